@@ -98,7 +98,9 @@ def parse_angle(value: Any) -> float:
     try:
         return float(text)
     except ValueError:
-        raise ValueError(f"not an angle: {value!r} (use rad, e.g. 1.57, '0.5pi', '-pi/2')") from None
+        raise ValueError(
+            f"not an angle: {value!r} (use rad, e.g. 1.57, '0.5pi', '-pi/2')"
+        ) from None
 
 
 def read_table(path: str | Path) -> dict[str, Any]:

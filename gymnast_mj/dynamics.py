@@ -12,6 +12,7 @@ All functions broadcast over numpy arrays; angles in rad, rates in rad/s, P0 in 
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,8 +42,9 @@ class InertiaConstants:
     k8: float
 
     @classmethod
+    @functools.lru_cache(maxsize=256)
     def of(cls, p: GymnastParams) -> InertiaConstants:
-        """Compute the constants for parameters ``p``."""
+        """The constants for parameters ``p`` (cached: params are frozen)."""
         return cls(
             m0=p.M + p.m1 + p.m2,
             Ja=p.J + p.J1 + p.J2,

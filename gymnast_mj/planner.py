@@ -20,6 +20,7 @@ can return to 0 in the sense -s. The plan with the smaller T is returned.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -39,7 +40,7 @@ from gymnast_mj.reduced import ReducedSystem
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
 PANEL_SWING_RAD = 0.5
 
-# Relative slack [-] for a switch that lands exactly on a phase boundary (zero-length phase).
+# Relative slack [-] below which a phase counts as zero-length (rounding of the inputs).
 _FEASIBILITY_SLACK = 1e-12
 
 
@@ -93,12 +94,17 @@ class Plan:
     turns: int
     theta_t1: float
     alternatives: tuple[Plan, ...] = ()
-    _reduced: ReducedSystem = dataclasses.field(default=None, repr=False, compare=False)  # type: ignore[assignment]
+
+    @functools.cached_property
+    def reduced(self) -> ReducedSystem:
+        """The reduced system (h1, h2 of eq. 15-19) about this plan's target joint angles."""
+        k = InertiaConstants.of(self.params)
+        return ReducedSystem.at_target(k, self.xr[0], self.xr[1], self.P0, self.u_max)
 
     @property
     def direction(self) -> int:
         """Sense s = +1 or -1 of the phase-2 joint rates."""
-        return 1 if self.phases[1].u1 > 0 or (self.phases[1].u1 == 0 and self.eta_switch >= 0) else -1
+        return 1 if self.phases[1].u1 > 0 else -1
 
     @property
     def switch_times(self) -> tuple[float, float]:
@@ -120,7 +126,7 @@ class Plan:
     def x(self, t: ArrayLike) -> NDArray[np.float64]:
         """Predicted state (psi1, psi2, theta) [rad] at times t [s], shape t.shape + (3,)."""
         t = self._checked_times(t)
-        red = self._reduced
+        red = self.reduced
         s = self.direction
         psi_r = np.array(self.xr[:2])
         theta_r = self.x_final[2]
@@ -131,8 +137,8 @@ class Plan:
 
         first = t < self.t1
         phase1 = self.phases[0]
-        u1 = np.array([phase1.u1, phase1.u2])
-        out[first, :2] = np.array(self.x0[:2]) + t[first, None] * u1
+        u1 = (phase1.u1, phase1.u2)
+        out[first, :2] = np.array(self.x0[:2]) + t[first, None] * np.array(u1)
         out[first, 2] = self.x0[2] + _phase1_rotation(
             InertiaConstants.of(self.params), self.x0[:2], u1, self.P0, t[first], self.t1
         )
@@ -225,33 +231,36 @@ def plan(
     k = InertiaConstants.of(params)
     q1, q2 = x0[0] - xr[0], x0[1] - xr[1]
     gap = q2 - q1
+    if abs(gap) <= _FEASIBILITY_SLACK * (1.0 + abs(q1) + abs(q2)):
+        gap = 0.0  # equal up to rounding: no phase 1
     sense = math.copysign(1.0, gap) if gap != 0.0 else 0.0
-    u_phase1 = np.array([sense * u_max, -sense * u_max])
+    u_phase1 = (sense * u_max, -sense * u_max)
     t1 = abs(gap) / (2.0 * u_max)
     eta1 = 0.5 * (q1 + q2)
     theta_t1 = x0[2] + float(_phase1_rotation(k, x0[:2], u_phase1, P0, np.array(t1), t1))
     red = ReducedSystem.at_target(k, xr[0], xr[1], P0, u_max)
 
-    turns = np.arange(-extra_turns, extra_turns + 1)
-    s = np.repeat([1.0, -1.0], turns.size)
-    j = np.tile(turns, 2)
-    q3_t1 = theta_t1 - (xr[2] + 2.0 * math.pi * j)
-    eta_s = red.F_inverse(s * u_max * (red.H(eta1, s) - q3_t1) / (2.0 * red.m0P0))
-    slack = _FEASIBILITY_SLACK * (1.0 + abs(eta1) + np.abs(eta_s))
-    lower = np.maximum(s * eta1, 0.0)  # s * eta_s must be at least this
-    feasible = s * eta_s >= lower - slack
-    eta_s = np.where(feasible, s * np.maximum(s * eta_s, lower), eta_s)
-    T = t1 + (np.abs(eta_s - eta1) + np.abs(eta_s)) / u_max
-    if not np.any(feasible):
+    candidates = []  # (T, direction s, eta(t2), turns j), one per feasible branch
+    for j in range(-extra_turns, extra_turns + 1):
+        q3_t1 = theta_t1 - (xr[2] + 2.0 * math.pi * j)
+        for s in (1.0, -1.0):
+            eta_s = red.F_inverse(s * u_max * (red.H(eta1, s) - q3_t1) / (2.0 * red.m0P0))
+            lower = max(s * eta1, 0.0)  # s * eta_s must reach this: phase 2 goes +s, phase 3 -s
+            if s * eta_s < lower - _FEASIBILITY_SLACK * (1.0 + abs(eta1) + abs(eta_s)):
+                continue
+            eta_s = s * max(s * eta_s, lower)
+            candidates.append((t1 + (abs(eta_s - eta1) + abs(eta_s)) / u_max, s, eta_s, j))
+    if not candidates:
         raise UnreachableTargetError(_unreachable_message(red, eta1, theta_t1, xr[2], P0, u_max))
 
-    order = [i for i in np.argsort(T, kind="stable") if feasible[i]]
+    candidates.sort(key=lambda c: c[0])
     plans = [
-        _make_plan(params, P0, u_max, x0, xr, t1, u_phase1, float(s[i]), float(eta_s[i]),
-                   eta1, int(j[i]), theta_t1, red)
-        for i in order
+        _make_plan(params, P0, u_max, x0, xr, t1, u_phase1, s, eta_s, eta1, j, theta_t1, ())
+        for _, s, eta_s, j in candidates[1:]
     ]
-    return dataclasses.replace(plans[0], alternatives=tuple(plans[1:]))
+    _, s, eta_s, j = candidates[0]
+    return _make_plan(params, P0, u_max, x0, xr, t1, u_phase1, s, eta_s, eta1, j, theta_t1,
+                      tuple(plans))
 
 
 def _make_plan(
@@ -261,43 +270,48 @@ def _make_plan(
     x0: tuple[float, float, float],
     xr: tuple[float, float, float],
     t1: float,
-    u_phase1: NDArray[np.float64],
+    u_phase1: tuple[float, float],
     s: float,
     eta_s: float,
     eta1: float,
     turns: int,
     theta_t1: float,
-    red: ReducedSystem,
+    alternatives: tuple[Plan, ...],
 ) -> Plan:
     t2 = t1 + abs(eta_s - eta1) / u_max
     T = t2 + abs(eta_s) / u_max
     rate = s * u_max
     phases = (
-        Phase(0.0, t1, float(u_phase1[0]), float(u_phase1[1])),
+        Phase(0.0, t1, u_phase1[0], u_phase1[1]),
         Phase(t1, t2, rate, rate),
         Phase(t2, T, -rate, -rate),
     )
     return Plan(params, P0, u_max, x0, xr, t1, t2, T, phases, eta_s, turns, theta_t1,
-                _reduced=red)
+                alternatives)
 
 
 def _phase1_rotation(
     k: InertiaConstants,
     psi0: Sequence[float],
-    u: NDArray[np.float64],
+    u: Sequence[float],
     P0: float,
     t: NDArray[np.float64],
     t_phase: float,
 ) -> NDArray[np.float64]:
-    """Body rotation theta(t) - theta(0) [rad] under constant joint rates u, for 0 <= t <= t_phase."""
-    swing = 2.0 * abs(float(u[0])) * t_phase
-    panels = max(1, math.ceil(swing / PANEL_SWING_RAD))
-    edges = np.arange(panels)[:, None]
-    fractions = ((edges + 0.5 * (_GL_NODES + 1.0)) / panels).ravel()
-    weights = np.tile(_GL_WEIGHTS, panels) / (2.0 * panels)
+    """Body rotation theta(t) - theta(0) [rad] under joint rates u held for 0 <= t <= t_phase."""
+    swing = 2.0 * abs(u[0]) * t_phase
+    fractions, weights = _composite_rule(max(1, math.ceil(swing / PANEL_SWING_RAD)))
     times = np.asarray(t, dtype=float)[..., None] * fractions
     rate = body_rate(k, psi0[0] + u[0] * times, psi0[1] + u[1] * times, u[0], u[1], P0)
     return np.asarray(t, dtype=float) * (rate @ weights)
+
+
+@functools.lru_cache(maxsize=64)
+def _composite_rule(panels: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Nodes in [0, 1] and weights of a composite Gauss-Legendre rule with ``panels`` panels."""
+    edges = np.arange(panels)[:, None]
+    fractions = ((edges + 0.5 * (_GL_NODES + 1.0)) / panels).ravel()
+    return fractions, np.tile(_GL_WEIGHTS, panels) / (2.0 * panels)
 
 
 def _unreachable_message(

@@ -4,7 +4,8 @@ With both joints at psi_i = psi_ir + eta moving together at u = s * u_max (s = +
 body-angle error q3 follows dq3/deta = 1/2 + c_s / D(eta), where
 
     D(eta) = W3 + W1 sin(eta) + W2 cos(eta)      (m0 times the system inertia, > 0)
-    c_s    = s m0 P0 / u_max + N0 - W3 / 2       (N0: m0 J1 + m0 J2 + k4 + k5 + 2 k8 cos(psi1r - psi2r))
+    c_s    = s m0 P0 / u_max + N0 - W3 / 2
+    N0     = m0 J1 + m0 J2 + k4 + k5 + 2 k8 cos(psi1r - psi2r)
 
 so q3 = H_s(eta) + const with H_s(eta) = eta / 2 + c_s F(eta) and F(eta) = integral_0^eta dp / D(p).
 ``H_{-1}`` is the paper's h1 and ``H_{+1}`` its h2 (eq. 15-19, with the m0 that the paper drops
@@ -17,11 +18,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from types import ModuleType
+from typing import TypeVar
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from gymnast_mj.dynamics import InertiaConstants
+
+Real = TypeVar("Real", float, NDArray[np.float64])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,6 +38,8 @@ class ReducedSystem:
         N0: eta-independent part of m0 (J1 + J2) + b + c on the surface [kg^2 m^2].
         m0P0: m0 times the angular momentum [kg^2 m^2 / s].
         u_max: joint-rate bound [rad/s].
+
+    Methods take a Python float (evaluated with ``math``, fast for the planner) or a numpy array.
     """
 
     W1: float
@@ -61,42 +68,45 @@ class ReducedSystem:
     def _sqrt_discriminant(self) -> float:
         return math.sqrt(self.W3**2 - self.W1**2 - self.W2**2)
 
-    def slope_coefficient(self, direction: ArrayLike) -> NDArray[np.float64]:
+    def slope_coefficient(self, direction: Real) -> Real:
         """c_s for joint direction s = +-1: H_s(eta) = eta/2 + c_s F(eta) [kg^2 m^2]."""
-        s = np.asarray(direction, dtype=float)
-        return s * self.m0P0 / self.u_max + self.N0 - 0.5 * self.W3
+        return direction * self.m0P0 / self.u_max + self.N0 - 0.5 * self.W3
 
-    def D(self, eta: ArrayLike) -> NDArray[np.float64]:
+    def D(self, eta: Real) -> Real:
         """D(eta) = W3 + W1 sin(eta) + W2 cos(eta) [kg^2 m^2]."""
-        eta = np.asarray(eta, dtype=float)
-        return self.W3 + self.W1 * np.sin(eta) + self.W2 * np.cos(eta)
+        lib = _lib(eta)
+        return self.W3 + self.W1 * lib.sin(eta) + self.W2 * lib.cos(eta)
 
-    def F(self, eta: ArrayLike) -> NDArray[np.float64]:
+    def F(self, eta: Real) -> Real:
         """F(eta) = integral_0^eta dp / D(p) [1 / (kg^2 m^2)], continuous for all real eta."""
-        eta = np.asarray(eta, dtype=float)
+        lib = _lib(eta)
         S = self._sqrt_discriminant
-        branch = np.round(eta / (2.0 * np.pi))
-        half = 0.5 * eta - branch * np.pi
-        angle = np.arctan(((self.W3 - self.W2) * np.tan(half) + self.W1) / S) + branch * np.pi
+        branch = lib.floor(eta / (2.0 * math.pi) + 0.5)
+        half = 0.5 * eta - branch * math.pi
+        angle = lib.atan(((self.W3 - self.W2) * lib.tan(half) + self.W1) / S) + branch * math.pi
         return 2.0 / S * (angle - math.atan(self.W1 / S))
 
-    def F_inverse(self, value: ArrayLike) -> NDArray[np.float64]:
+    def F_inverse(self, value: Real) -> Real:
         """The eta [rad] with F(eta) = value (F is strictly increasing and onto)."""
-        value = np.asarray(value, dtype=float)
+        lib = _lib(value)
         S = self._sqrt_discriminant
         angle = 0.5 * S * value + math.atan(self.W1 / S)
-        branch = np.round(angle / np.pi)
-        tan_half = (S * np.tan(angle - branch * np.pi) - self.W1) / (self.W3 - self.W2)
-        return 2.0 * (np.arctan(tan_half) + branch * np.pi)
+        branch = lib.floor(angle / math.pi + 0.5)
+        tan_half = (S * lib.tan(angle - branch * math.pi) - self.W1) / (self.W3 - self.W2)
+        return 2.0 * (lib.atan(tan_half) + branch * math.pi)
 
-    def H(self, eta: ArrayLike, direction: ArrayLike) -> NDArray[np.float64]:
+    def H(self, eta: Real, direction: Real) -> Real:
         """H_s(eta) [rad]: body-angle change from eta = 0 to eta moving at u = s u_max.
 
         ``H(eta, -1)`` is the paper's h1, ``H(eta, +1)`` its h2; both vanish at eta = 0.
         """
-        eta = np.asarray(eta, dtype=float)
         return 0.5 * eta + self.slope_coefficient(direction) * self.F(eta)
 
-    def H_integrand(self, eta: ArrayLike, direction: ArrayLike) -> NDArray[np.float64]:
+    def H_integrand(self, eta: Real, direction: Real) -> Real:
         """dH_s/deta = 1/2 + c_s / D(eta) [-], the integrand of eq. (15) and (19)."""
         return 0.5 + self.slope_coefficient(direction) / self.D(eta)
+
+
+def _lib(x: object) -> ModuleType:
+    """``math`` for Python scalars (fast), ``numpy`` for arrays: one formula serves both."""
+    return math if isinstance(x, float | int) else np
