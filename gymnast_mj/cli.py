@@ -12,13 +12,16 @@ import json
 import os
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from gymnast_mj.case import DIVE, Case, load_case, load_params, parse_angle
 from gymnast_mj.errors import GymnastError
 from gymnast_mj.planner import Plan, plan
+from gymnast_mj.result import SimResult, Tolerances
 
 PROG = "gymnast-mj"
+EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
@@ -96,6 +99,114 @@ def _run_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def add_simulation_arguments(parser: argparse.ArgumentParser) -> None:
+    """MuJoCo settings, shared by the commands that simulate."""
+    group = parser.add_argument_group("simulation")
+    group.add_argument("--timestep", type=float, default=5e-4, metavar="S",
+                       help="largest MuJoCo step [s] (default 5e-4)")
+    group.add_argument("--integrator", default="RK4",
+                       help="RK4 (default), implicitfast, implicit or Euler")
+    group.add_argument("--bandwidth", type=float, default=None, metavar="RAD_S",
+                       help="servo natural frequency [rad/s] (default 50)")
+    group.add_argument("--no-feedforward", action="store_true",
+                       help="servos only: no inverse-dynamics torque")
+
+
+def simulate_case(args: argparse.Namespace) -> tuple[Plan, SimResult]:
+    """Plan the case the options describe and simulate it with the options' settings."""
+    from gymnast_mj.simulate import default_gains, simulate  # imports MuJoCo
+
+    p = plan_case(case_from_args(args))
+    gains = None if args.bandwidth is None else default_gains(p.params, p.x0[:2], args.bandwidth)
+    result = simulate(p, timestep=args.timestep, integrator=args.integrator, gains=gains,
+                      feedforward=not args.no_feedforward)
+    return p, result
+
+
+def format_agreement(result: SimResult, tolerances: Tolerances) -> str:
+    """The agreement table and the pass/fail line."""
+    lines = ["", "MuJoCo vs planner                 value        bound   ok"]
+    labels = {"final_error": "final error |x(T) - xr| [rad]",
+              "max_theta_deviation": "max |theta_mj - theta_plan| [rad]",
+              "model_error": "model error (eq. 3 on MuJoCo psi)",
+              "momentum_drift": "angular-momentum drift [-]",
+              "max_tilt": "out-of-plane tilt [rad]"}
+    for check in result.checks(tolerances):
+        lines.append(f"{labels[check.name]:<33} {check.value:9.2e}   {check.limit:8.1e}   "
+                     f"{'yes' if check.passed else 'NO'}")
+    torque, power = result.peak_torque, result.peak_power
+    lines += [f"{'peak torque shoulder/hip [N m]':<33} {torque[0]:9.1f} / {torque[1]:.1f}",
+              f"{'peak power shoulder/hip [W]':<33} {power[0]:9.1f} / {power[1]:.1f}",
+              f"{'steps, integrator':<33} {result.t.size - 1:9d}   "
+              f"{result.settings['integrator']} at <= {result.settings['timestep']:g} s", ""]
+    verdict = "PASS" if result.passed(tolerances) else "FAIL"
+    failed = [c.name for c in result.checks(tolerances) if not c.passed]
+    lines.append(f"{verdict}: MuJoCo " + ("agrees with the plan within every bound" if not failed
+                                         else f"misses {', '.join(failed)}"))
+    return "\n".join(lines)
+
+
+def _run_verify(args: argparse.Namespace) -> int:
+    p, result = simulate_case(args)
+    tolerances = Tolerances()
+    if args.save:
+        result.save(args.save)
+    if args.json:
+        print(json.dumps({"plan": p.to_dict(), **result.summary(),
+                          "passed": result.passed(tolerances)}, indent=2))
+    else:
+        print(format_plan(p))
+        print(format_agreement(result, tolerances))
+    return 0 if result.passed(tolerances) else EXIT_CHECK_FAILED
+
+
+def _run_figures(args: argparse.Namespace) -> int:
+    from gymnast_mj.figures import write_figures
+
+    p, result = simulate_case(args)
+    paths = write_figures(p, args.output, result=result, formats=tuple(args.format))
+    for path in paths:
+        print(path)
+    return 0
+
+
+def _run_render(args: argparse.Namespace) -> int:
+    from gymnast_mj.render import render
+
+    _, result = simulate_case(args)
+    path = render(result, args.output, fps=args.fps, width=args.width, height=args.height,
+                  slowmo=args.slowmo)
+    print(path)
+    return 0
+
+
+def _run_demo(args: argparse.Namespace) -> int:
+    """The main job: plan the case, verify it in MuJoCo, write the video and the figures."""
+    from gymnast_mj.figures import write_figures
+    from gymnast_mj.render import render
+
+    p, result = simulate_case(args)
+    tolerances = Tolerances()
+    print(format_plan(p))
+    print(format_agreement(result, tolerances))
+    out = Path(args.output)
+    video = render(result, out / "dive.mp4", fps=args.fps, width=args.width, height=args.height,
+                   slowmo=args.slowmo)
+    figures = write_figures(p, out / "figures", result=result)
+    saved = result.save(out / "dive.npz")
+    print(f"\nvideo:   {video}\nfigures: {', '.join(str(f) for f in figures)}\ndata:    {saved}")
+    return 0 if result.passed(tolerances) else EXIT_CHECK_FAILED
+
+
+def _add_video_arguments(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("video")
+    group.add_argument("--width", type=int, default=1280, help="frame width [px] (default 1280)")
+    group.add_argument("--height", type=int, default=720, help="frame height [px] (default 720)")
+    group.add_argument("--fps", type=float, default=60.0, help="frames per second (default 60)")
+    group.add_argument("--slowmo", type=float, default=1.0,
+                       help="slow-motion factor: 2 plays at half speed (default 1)")
+
+
 Command = Callable[[argparse.Namespace], int]
 
 
@@ -109,6 +220,36 @@ def build_parser() -> argparse.ArgumentParser:
     add_case_arguments(plan_parser)
     plan_parser.add_argument("--json", action="store_true", help="print the plan as JSON")
     plan_parser.set_defaults(run=_run_plan)
+
+    verify = sub.add_parser("verify", help="plan, simulate in MuJoCo, compare (exit 1 on fail)")
+    add_case_arguments(verify)
+    add_simulation_arguments(verify)
+    verify.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    verify.add_argument("--save", metavar="FILE.npz", help="also save the time series")
+    verify.set_defaults(run=_run_verify)
+
+    render = sub.add_parser("render", help="simulate and write a video (.mp4, or .gif)")
+    add_case_arguments(render)
+    add_simulation_arguments(render)
+    _add_video_arguments(render)
+    render.add_argument("-o", "--output", required=True, metavar="PATH", help="video file")
+    render.set_defaults(run=_run_render)
+
+    figures = sub.add_parser("figures", help="simulate and write the paper's figures")
+    add_case_arguments(figures)
+    add_simulation_arguments(figures)
+    figures.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
+    figures.add_argument("--format", nargs="+", default=["png"], choices=["png", "svg"],
+                         help="file format(s) (default png)")
+    figures.set_defaults(run=_run_figures)
+
+    demo = sub.add_parser("demo", help="plan the dive, verify it, write video and figures")
+    add_case_arguments(demo)
+    add_simulation_arguments(demo)
+    _add_video_arguments(demo)
+    demo.add_argument("-o", "--output", default="renders", metavar="DIR",
+                      help="output folder (default renders/)")
+    demo.set_defaults(run=_run_demo)
     return parser
 
 

@@ -123,6 +123,7 @@ def simulate(
     segments, switches = _schedule(plan, timestep)
     controls = [_segment_controls(plan, seg, switches, feedforward) for seg in segments]
     states, sensors = _run(model, data, segments, controls)
+    warnings = int(sum(warning.number for warning in data.warning))
 
     nq = model.nq
     qpos, qvel = states[:, 1 : 1 + nq], states[:, 1 + nq : 1 + nq + model.nv]
@@ -156,6 +157,7 @@ def simulate(
             "kp": list(gains.kp),
             "kv": list(gains.kv),
             "feedforward": feedforward,
+            "mujoco_warnings": warnings,
         },
         plan=plan.to_dict(),
     )

@@ -71,3 +71,49 @@ def test_importing_the_package_does_not_import_mujoco():
     code = "import sys, gymnast_mj; gymnast_mj.plan; print('mujoco' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_verify_passes_on_the_dive(capsys):
+    assert main(["verify"]) == 0
+    out = capsys.readouterr().out
+    assert "PASS" in out and "model error" in out and "t2 = 0.9628 s" in out
+
+
+def test_verify_json_and_save(tmp_path, capsys):
+    path = tmp_path / "dive.npz"
+    assert main(["verify", "--json", "--save", str(path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"final_error", "max_theta_deviation", "model_error", "momentum_drift"} <= set(data)
+    assert data["passed"] is True and path.exists()
+
+
+def test_verify_exit_1_on_failed_check(capsys):
+    assert main(["verify", "--integrator", "implicitfast"]) == 1
+    assert "FAIL" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "pattern"),
+    [(["verify", "--timestep", "0"], "timestep"),
+     (["verify", "--integrator", "magic"], "integrator"),
+     (["verify", "--bandwidth", "-5"], "bandwidth"),
+     (["verify", "--p0", "0"], "P0 = 0")],
+)
+def test_verify_bad_input_exit_2(capsys, argv, pattern):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and re.search(pattern, err[0])
+
+
+def test_figures_command(tmp_path, capsys):
+    assert main(["figures", "-o", str(tmp_path / "figs"), "--timestep", "2e-3"]) == 0
+    written = capsys.readouterr().out.split()
+    assert len(written) == 5 and all(tmp_path.joinpath("figs", w.split("/")[-1]).stat().st_size
+                                      for w in written)
+
+
+def test_figures_unwritable_folder(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["figures", "-o", str(blocker / "figs"), "--timestep", "2e-3"]) == 2
+    assert "cannot" in capsys.readouterr().err

@@ -2,7 +2,6 @@
 
 import math
 
-import mujoco
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -133,8 +132,5 @@ def test_bad_gains_and_plan(dive_plan):
         simulate({"t1": 0.1})
 
 
-def test_no_mujoco_warnings(dive_plan):
-    model = build_model(dive_plan.params)
-    data = mujoco.MjData(model)
-    simulate(dive_plan, model=model)
-    assert all(w.number == 0 for w in data.warning)
+def test_no_mujoco_warnings(dive_result):
+    assert dive_result.settings["mujoco_warnings"] == 0
