@@ -12,25 +12,15 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
+from timing import median_time
 
 from gymnast_mj import UnreachableTargetError, plan, state_derivative
 from gymnast_mj.case import DIVE, Case
 from gymnast_mj.sampling import reachable_random_cases
-
-
-def time_call(fn, repeats: int) -> float:
-    """Median wall time of fn() over ``repeats`` calls [s]."""
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
 
 
 def shooting_plan(case: Case) -> float:
@@ -83,13 +73,13 @@ def main() -> None:
         return plan(c.params, c.x0, c.xr, c.P0, c.u_max)
 
     cases = reachable_random_cases(args.cases, seed=7)
-    dive_us = time_call(lambda: plan_case(DIVE), 2000) * 1e6
-    random_us = statistics.median(time_call(lambda c=c: plan_case(c), 5) for c in cases) * 1e6
+    dive_us = median_time(lambda: plan_case(DIVE), 2000) * 1e6
+    random_us = statistics.median(median_time(lambda c=c: plan_case(c), 5) for c in cases) * 1e6
     subset = cases[: args.baseline_cases]
-    baseline = [time_call(lambda c=c: shooting_plan(c), 1) for c in subset]
+    baseline = [median_time(lambda c=c: shooting_plan(c), 1) for c in subset]
     agreement = max(abs(shooting_plan(c) - plan_case(c).T) for c in subset[:10])
     baseline_us = statistics.median(baseline) * 1e6
-    dive_baseline_us = time_call(lambda: shooting_plan(DIVE), 3) * 1e6
+    dive_baseline_us = median_time(lambda: shooting_plan(DIVE), 3) * 1e6
 
     print(f"plan() median latency, paper's dive:          {dive_us:10.1f} us")
     print(f"plan() median latency, {len(cases)} random cases:   {random_us:10.1f} us")

@@ -10,26 +10,16 @@ drift of Euler, implicitfast and RK4 at equal timestep: why the defaults are wha
 
 from __future__ import annotations
 
-import statistics
-import time
 import warnings
 
 import mujoco
 import numpy as np
+from timing import median_time
 
 from gymnast_mj import plan
 from gymnast_mj.case import DIVE
 from gymnast_mj.model import build_model
 from gymnast_mj.simulate import DEFAULT_BANDWIDTH, DEFAULT_TIMESTEP, default_gains, simulate
-
-
-def median_time(fn, repeats: int = 15) -> float:
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
 
 
 def row(label: str, result) -> str:
@@ -67,7 +57,7 @@ def main() -> None:
     print(f"\n== servo bandwidth (RK4, {DEFAULT_TIMESTEP:g} s), default {DEFAULT_BANDWIDTH:g}")
     print(header)
     for feedforward in (True, False):
-        for bandwidth in (10.0, 20.0, 50.0, 100.0, 200.0):
+        for bandwidth in (10.0, 20.0, 30.0, 50.0, 100.0, 200.0):
             gains = default_gains(p.params, p.x0[:2], bandwidth)
             label = f"{bandwidth:g} rad/s, ff {'on' if feedforward else 'off'}"
             with warnings.catch_warnings():

@@ -107,7 +107,7 @@ def add_simulation_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--integrator", default="RK4",
                        help="RK4 (default), implicitfast, implicit or Euler")
     group.add_argument("--bandwidth", type=float, default=None, metavar="RAD_S",
-                       help="servo natural frequency [rad/s] (default 50)")
+                       help="servo natural frequency [rad/s] (default 30)")
     group.add_argument("--no-feedforward", action="store_true",
                        help="servos only: no inverse-dynamics torque")
 

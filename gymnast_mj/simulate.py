@@ -46,7 +46,7 @@ from gymnast_mj.result import SimResult
 DEFAULT_TIMESTEP = 5e-4
 """Largest simulation step [s]."""
 DEFAULT_INTEGRATOR = "RK4"
-DEFAULT_BANDWIDTH = 50.0
+DEFAULT_BANDWIDTH = 30.0
 """Servo natural frequency [rad/s], critically damped, of the default gains (bench_sim.py)."""
 
 SWITCH_SUBSTEPS = 8
