@@ -174,7 +174,8 @@ def _run_render(args: argparse.Namespace) -> int:
     from gymnast_mj.render import render
 
     _, result = simulate_case(args)
-    path = render(result, args.output, fps=args.fps, width=args.width, height=args.height,
+    fps = args.fps or (25.0 if str(args.output).lower().endswith(".gif") else 60.0)
+    path = render(result, args.output, fps=fps, width=args.width, height=args.height,
                   slowmo=args.slowmo)
     print(path)
     return 0
@@ -190,8 +191,8 @@ def _run_demo(args: argparse.Namespace) -> int:
     print(format_plan(p))
     print(format_agreement(result, tolerances))
     out = Path(args.output)
-    video = render(result, out / "dive.mp4", fps=args.fps, width=args.width, height=args.height,
-                   slowmo=args.slowmo)
+    video = render(result, out / "dive.mp4", fps=args.fps or 60.0, width=args.width,
+                   height=args.height, slowmo=args.slowmo)
     figures = write_figures(p, out / "figures", result=result)
     saved = result.save(out / "dive.npz")
     print(f"\nvideo:   {video}\nfigures: {', '.join(str(f) for f in figures)}\ndata:    {saved}")
@@ -202,7 +203,8 @@ def _add_video_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("video")
     group.add_argument("--width", type=int, default=1280, help="frame width [px] (default 1280)")
     group.add_argument("--height", type=int, default=720, help="frame height [px] (default 720)")
-    group.add_argument("--fps", type=float, default=60.0, help="frames per second (default 60)")
+    group.add_argument("--fps", type=float, default=None,
+                       help="frames per second (default 60; 25 for a GIF)")
     group.add_argument("--slowmo", type=float, default=1.0,
                        help="slow-motion factor: 2 plays at half speed (default 1)")
 

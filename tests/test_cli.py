@@ -117,3 +117,10 @@ def test_figures_unwritable_folder(tmp_path, capsys):
     blocker.write_text("x")
     assert main(["figures", "-o", str(blocker / "figs"), "--timestep", "2e-3"]) == 2
     assert "cannot" in capsys.readouterr().err
+
+
+def test_render_gif_defaults_to_a_gif_frame_rate(tmp_path, capsys):
+    path = tmp_path / "dive.gif"
+    assert main(["render", "-o", str(path), "--width", "160", "--height", "96",
+                 "--timestep", "2e-3"]) == 0
+    assert path.stat().st_size > 0
