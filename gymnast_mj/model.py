@@ -207,6 +207,14 @@ def _remap_x(body: mujoco.MjsBody, fn: Callable[[float], float]) -> None:
             fromto[3] = fn(float(fromto[3]))
 
 
+def integrator_enum(name: str) -> mujoco.mjtIntegrator:
+    """The MuJoCo integrator called ``name`` (one of ``INTEGRATORS``, any case)."""
+    for key, value in INTEGRATORS.items():
+        if key.lower() == str(name).lower():
+            return value
+    raise InvalidInputError(f"unknown integrator {name!r} (use one of {', '.join(INTEGRATORS)})")
+
+
 def build_model(
     params: GymnastParams,
     *,
@@ -237,14 +245,7 @@ def build_model(
             ) from None
         if not (math.isfinite(timestep) and timestep > 0.0):
             raise InvalidInputError(f"timestep must be finite and > 0 s, got {timestep!r}")
-    mj_integrator = None
-    if integrator is not None:
-        matches = [v for k, v in INTEGRATORS.items() if k.lower() == str(integrator).lower()]
-        if not matches:
-            raise InvalidInputError(
-                f"unknown integrator {integrator!r} (use one of {', '.join(INTEGRATORS)})"
-            )
-        mj_integrator = matches[0]
+    mj_integrator = None if integrator is None else integrator_enum(integrator)
 
     spec = build_spec(params, scene=scene)
     if gains is not None:

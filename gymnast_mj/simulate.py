@@ -31,12 +31,12 @@ from gymnast_mj.dynamics import body_rate
 from gymnast_mj.errors import InvalidInputError, ModelMismatchError
 from gymnast_mj.inverse_dynamics import constant_rate_torque, mass_matrix, switch_impulse
 from gymnast_mj.model import (
-    INTEGRATORS,
     PLANE_NORMAL,
     TORSO_QUAT0,
     ModelIndex,
     ServoGains,
     build_model,
+    integrator_enum,
     params_from_model,
 )
 from gymnast_mj.params import GymnastParams
@@ -163,13 +163,6 @@ def simulate(
     )
 
 
-def _integrator(name: str) -> mujoco.mjtIntegrator:
-    for key, value in INTEGRATORS.items():
-        if key.lower() == str(name).lower():
-            return value
-    raise InvalidInputError(f"unknown integrator {name!r} (use one of {', '.join(INTEGRATORS)})")
-
-
 def _check_model_fits(model: mujoco.MjModel, params: GymnastParams) -> None:
     found = params_from_model(model)
     wrong = [
@@ -198,7 +191,7 @@ def _with_settings(
         model.actuator_gainprm[actuator, 0] = kv
         model.actuator_biasprm[actuator, 1:3] = (0.0, -kv)
     model.opt.timestep = timestep
-    model.opt.integrator = _integrator(integrator)
+    model.opt.integrator = integrator_enum(integrator)
     return model
 
 
@@ -338,8 +331,7 @@ def _plane_angle(
     rx = w0 * x - x0 * w - y0 * z + z0 * y
     ry = w0 * y + x0 * z - y0 * w - z0 * x
     rz = w0 * z - x0 * y + y0 * x - z0 * w
-    theta = np.unwrap(2.0 * np.arctan2(rz, rw), period=4.0 * np.pi)
-    theta = np.unwrap(theta)
+    theta = np.unwrap(2.0 * np.arctan2(rz, rw))  # also removes the q / -q double cover
     theta += 2.0 * np.pi * np.round((theta0 - theta[0]) / (2.0 * np.pi))
     tilt = 2.0 * np.arctan2(np.hypot(rx, ry), np.hypot(rw, rz))
     return theta, tilt
